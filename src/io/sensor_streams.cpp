@@ -77,14 +77,15 @@ template <class T>
 void normalizeTimeline(std::vector<T>& rows, const std::string& series, const TimelinePolicy& policy,
                        ReadTally& tally, TimelineReport& report) {
   const auto max_back_ns = static_cast<std::int64_t>(policy.max_backwards_s * 1e9);
-  std::vector<T> kept;
-  kept.reserve(rows.size());
+  // In place: rows [0, kept) are the rows kept so far (no second copy of a long series).
+  std::size_t kept = 0;
   std::int64_t latest = 0;
   bool sorted = true;
   std::size_t out_of_order = 0;  // kept, so not a skip: noted once
-  for (T& r : rows) {
-    if (!kept.empty()) {
-      const T& prev = kept.back();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    T& r = rows[i];
+    if (kept > 0) {
+      const T& prev = rows[kept - 1];
       if (r.t_ns == prev.t_ns) {
         tally.skip(sameValues(r, prev) ? "duplicate row" : "duplicate time", r.line, series);
         ++report.dropped_rows;
@@ -101,26 +102,27 @@ void normalizeTimeline(std::vector<T>& rows, const std::string& series, const Ti
         sorted = false;
       }
     }
-    latest = kept.empty() ? r.t_ns : std::max(latest, r.t_ns);
-    kept.push_back(std::move(r));
+    latest = kept == 0 ? r.t_ns : std::max(latest, r.t_ns);
+    if (kept != i) rows[kept] = std::move(r);
+    ++kept;
   }
+  rows.resize(kept);
   if (!sorted) {
     tally.notes.push_back(series + ": " + std::to_string(out_of_order) + " rows out of order, sorted");
-    std::stable_sort(kept.begin(), kept.end(), [](const T& a, const T& b) { return a.t_ns < b.t_ns; });
+    std::stable_sort(rows.begin(), rows.end(), [](const T& a, const T& b) { return a.t_ns < b.t_ns; });
     // Sorting may have brought equal times together.
-    std::vector<T> unique;
-    unique.reserve(kept.size());
-    for (T& r : kept) {
-      if (!unique.empty() && unique.back().t_ns == r.t_ns) {
-        tally.skip("duplicate time", r.line, series);
+    std::size_t unique = 0;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (unique > 0 && rows[unique - 1].t_ns == rows[i].t_ns) {
+        tally.skip("duplicate time", rows[i].line, series);
         ++report.dropped_rows;
         continue;
       }
-      unique.push_back(std::move(r));
+      if (unique != i) rows[unique] = std::move(rows[i]);
+      ++unique;
     }
-    kept = std::move(unique);
+    rows.resize(unique);
   }
-  rows = std::move(kept);
   reportGapsAndRates(rows, series, policy, tally, report);
 }
 
@@ -228,6 +230,19 @@ void computeAttitude(std::vector<SensorSample>& samples) {
     samples[i].roll_deg = att[i].roll_deg;
 }
 
+// The merge frees the rows it has passed as it goes, so that the streams' memory goes down while
+// the merged samples' goes up (instead of both being whole at the end): every kDropCheckRows
+// samples, a stream of which at least a quarter (and kDropMinRows rows) lies before its current
+// index is copied without those rows. Indexes are shifted accordingly; the values are unchanged.
+constexpr std::size_t kDropCheckRows = 4096;
+constexpr std::size_t kDropMinRows = 65536;
+template <class T>
+void dropPassed(std::vector<T>& rows, std::size_t& i) {
+  if (i < kDropMinRows || i < rows.size() / 4) return;
+  std::vector<T>(rows.begin() + static_cast<std::ptrdiff_t>(i), rows.end()).swap(rows);
+  i = 0;
+}
+
 }  // namespace
 
 MergedSensors mergeSensorStreams(SensorStreams s, const std::string& file, const TimelinePolicy& policy,
@@ -243,9 +258,11 @@ MergedSensors mergeSensorStreams(SensorStreams s, const std::string& file, const
   const auto max_gap_ns = static_cast<std::int64_t>(policy.max_interpolation_gap_s * 1e9);
   const bool compute_attitude = s.attitude.empty() && !s.mag_uT.empty();
   out.attitude_computed = compute_attitude && !s.accel_mps2.empty();
-  std::size_t ig = 0, im = 0, io = 0, ip = 0;
+  std::size_t ia = 0, ig = 0, im = 0, io = 0, ip = 0;
   out.series.samples.reserve(s.accel_mps2.size());
-  for (const TimedVec3& a : s.accel_mps2) {
+  std::size_t since_drop = 0;
+  while (ia < s.accel_mps2.size()) {
+    const TimedVec3 a = s.accel_mps2[ia++];
     SensorSample x;
     x.time = UtcTime{a.t_ns};
     x.accel_body_mps2 = a.v;
@@ -272,6 +289,14 @@ MergedSensors mergeSensorStreams(SensorStreams s, const std::string& file, const
       if (std::llabs(s.pressure_hPa[best].t_ns - a.t_ns) <= kNsPerS) x.pressure_hPa = s.pressure_hPa[best].value;
     }
     out.series.samples.push_back(x);
+    if (++since_drop == kDropCheckRows) {
+      since_drop = 0;
+      dropPassed(s.accel_mps2, ia);
+      dropPassed(s.gyro_radps, ig);
+      dropPassed(s.mag_uT, im);
+      dropPassed(s.attitude, io);
+      dropPassed(s.pressure_hPa, ip);
+    }
   }
   if (compute_attitude) computeAttitude(out.series.samples);
   return out;
