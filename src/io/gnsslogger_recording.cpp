@@ -12,83 +12,131 @@ namespace {
 
 constexpr std::int64_t kNsPerMs = 1'000'000;
 
+// What the sensor and Fix lines leave while the log streams by: the sensor streams themselves
+// (the lines are not kept). Which of a calibrated or Uncal series is used, and the boot clock's
+// offset to UTC, are known only at the end of the log: each kind has its own stream, and a row's
+// time stays on the boot clock (flagged) until the offset is known.
+constexpr std::size_t kKinds = 7;  // GnssLoggerSensor
 struct Collected {
-  // Per sensor kind, as read (clock not yet resolved).
-  std::vector<GnssLoggerSensorLine> sensors;
+  std::vector<TimedVec3> vec[kKinds];  // Accel ... UncalMag (value minus bias for Uncal*)
+  std::vector<TimedAttitude> attitude;  // OrientationDeg
+  // Per row of each stream: t_ns is elapsedRealtimeNanos (boot clock, offset added at the end)
+  // rather than utcTimeMillis (UTC already).
+  std::vector<bool> on_boot_clock[kKinds];
+  bool has[kKinds] = {};
+  std::size_t sensor_lines = 0;
+  // utcTimeMillis - elapsedRealtimeNanos of the sensor lines that have both (the phone's estimate).
+  std::vector<std::int64_t> phone;
   std::vector<GnssLoggerFix> fixes;
   // The log's NMEA lines, decoded as they stream by (only their sentences are kept).
   std::unique_ptr<NmeaLineReader> nmea;
 };
-
-std::int64_t median(std::vector<std::int64_t> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-ClockOffset offset(const std::string& method, const std::vector<std::int64_t>& v) {
-  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-  const std::int64_t m = median(v);
-  return ClockOffset{"sensors", "elapsedRealtimeNanos", method, static_cast<double>(m) * 1e-9,
-                     static_cast<double>(*hi - *lo) * 1e-9, v.size(), m};
-}
-
-// UTC = elapsedRealtimeNanos + offset. Best: the GPS fixes, whose UnixTimeMillis is GNSS time and
-// whose elapsedRealtimeNanos is the same instant on the boot clock. Else the sensor lines'
-// utcTimeMillis, the phone's own (NTP) estimate of boot time, to the millisecond.
-std::optional<ClockOffset> bootClockOffset(const Collected& c, std::vector<std::string>& notes) {
-  std::vector<std::int64_t> gnss, phone;
-  // Only the GNSS chipset's fixes carry GNSS time; fused and network ones carry the phone's.
-  for (const GnssLoggerFix& f : c.fixes)
-    if (f.provider == "GPS" && f.elapsed_realtime_ns) gnss.push_back(f.fix.time.unix_ns - *f.elapsed_realtime_ns);
-  for (const GnssLoggerSensorLine& s : c.sensors)
-    if (s.utc_ms && s.elapsed_ns) phone.push_back(*s.utc_ms * kNsPerMs - *s.elapsed_ns);
-  if (!gnss.empty() && !phone.empty()) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "phone clock (utcTimeMillis) minus GNSS time: %+.3f s",
-                  static_cast<double>(median(phone) - median(gnss)) * 1e-9);
-    notes.push_back(buf);
-  }
-  if (!gnss.empty()) return offset("Fix GPS: UnixTimeMillis - elapsedRealtimeNanos (median)", gnss);
-  if (!phone.empty()) return offset("utcTimeMillis - elapsedRealtimeNanos (median)", phone);
-  return std::nullopt;
-}
-
-std::int64_t sensorTime_ns(const GnssLoggerSensorLine& s, const std::optional<ClockOffset>& boot) {
-  if (s.elapsed_ns && boot) return *s.elapsed_ns + boot->offset_ns;
-  return s.utc_ms ? *s.utc_ms * kNsPerMs : 0;
-}
 
 Vec3 corrected(const GnssLoggerSensorLine& s) {
   if (!s.bias.present()) return s.value;
   return {s.value.x - s.bias.x, s.value.y - s.bias.y, s.value.z - s.bias.z};
 }
 
+// The calibrated kind and its Uncal* twin, as pairs of indexes.
+constexpr std::size_t kPairs[3][2] = {
+    {static_cast<std::size_t>(GnssLoggerSensor::kAccel), static_cast<std::size_t>(GnssLoggerSensor::kUncalAccel)},
+    {static_cast<std::size_t>(GnssLoggerSensor::kGyro), static_cast<std::size_t>(GnssLoggerSensor::kUncalGyro)},
+    {static_cast<std::size_t>(GnssLoggerSensor::kMag), static_cast<std::size_t>(GnssLoggerSensor::kUncalMag)}};
+std::size_t uncalOf(std::size_t k) {
+  for (const auto& p : kPairs)
+    if (p[0] == k) return p[1];
+  return kKinds;
+}
+std::size_t calibratedOf(std::size_t k) {
+  for (const auto& p : kPairs)
+    if (p[1] == k) return p[0];
+  return kKinds;
+}
+
+void collect(Collected& c, const GnssLoggerSensorLine& s) {
+  ++c.sensor_lines;
+  const auto k = static_cast<std::size_t>(s.kind);
+  // A calibrated line makes its Uncal* stream unused (toStreams): not kept from then on.
+  if (const std::size_t u = uncalOf(k); u < kKinds && !c.has[k]) {
+    std::vector<TimedVec3>().swap(c.vec[u]);
+    std::vector<bool>().swap(c.on_boot_clock[u]);
+  }
+  c.has[k] = true;
+  if (!s.elapsed_ns && !s.utc_ms) return;
+  if (s.utc_ms && s.elapsed_ns) c.phone.push_back(*s.utc_ms * kNsPerMs - *s.elapsed_ns);
+  if (const std::size_t cal = calibratedOf(k); cal < kKinds && c.has[cal]) return;
+  const std::int64_t t = s.elapsed_ns ? *s.elapsed_ns : *s.utc_ms * kNsPerMs;
+  c.on_boot_clock[k].push_back(s.elapsed_ns.has_value());
+  if (s.kind == GnssLoggerSensor::kOrientation)
+    c.attitude.push_back({t, s.value.x, s.value.y, s.value.z, s.line});
+  else
+    c.vec[k].push_back({t, corrected(s), s.line});
+}
+
+// Sorts v (in place: the phone's values are one per sensor line).
+ClockOffset offset(const std::string& method, std::vector<std::int64_t>& v) {
+  std::sort(v.begin(), v.end());
+  const std::int64_t m = v[v.size() / 2];
+  return ClockOffset{"sensors", "elapsedRealtimeNanos", method, static_cast<double>(m) * 1e-9,
+                     static_cast<double>(v.back() - v.front()) * 1e-9, v.size(), m};
+}
+
+// UTC = elapsedRealtimeNanos + offset. Best: the GPS fixes, whose UnixTimeMillis is GNSS time and
+// whose elapsedRealtimeNanos is the same instant on the boot clock. Else the sensor lines'
+// utcTimeMillis, the phone's own (NTP) estimate of boot time, to the millisecond.
+std::optional<ClockOffset> bootClockOffset(Collected& c, std::vector<std::string>& notes) {
+  std::vector<std::int64_t> gnss;
+  std::vector<std::int64_t>& phone = c.phone;
+  // Only the GNSS chipset's fixes carry GNSS time; fused and network ones carry the phone's.
+  for (const GnssLoggerFix& f : c.fixes)
+    if (f.provider == "GPS" && f.elapsed_realtime_ns) gnss.push_back(f.fix.time.unix_ns - *f.elapsed_realtime_ns);
+  std::optional<ClockOffset> gnss_offset, phone_offset;
+  if (!gnss.empty()) gnss_offset = offset("Fix GPS: UnixTimeMillis - elapsedRealtimeNanos (median)", gnss);
+  if (!phone.empty()) phone_offset = offset("utcTimeMillis - elapsedRealtimeNanos (median)", phone);
+  std::vector<std::int64_t>().swap(phone);
+  if (gnss_offset && phone_offset) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "phone clock (utcTimeMillis) minus GNSS time: %+.3f s",
+                  static_cast<double>(phone_offset->offset_ns - gnss_offset->offset_ns) * 1e-9);
+    notes.push_back(buf);
+  }
+  return gnss_offset ? gnss_offset : phone_offset;
+}
+
+// Rows on the boot clock get the offset (time 0 without one: such a row has no utcTimeMillis
+// either, or there would be an offset).
+template <class T>
+void toUtc(std::vector<T>& rows, const std::vector<bool>& on_boot_clock, const std::optional<ClockOffset>& boot) {
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (on_boot_clock[i]) rows[i].t_ns = boot ? rows[i].t_ns + boot->offset_ns : 0;
+}
+
 // Calibrated lines when the log has them, else the uncalibrated ones minus their bias (what
-// Android's calibrated sensor reports).
-SensorStreams toStreams(const Collected& c, const std::optional<ClockOffset>& boot, std::vector<std::string>& notes) {
-  bool has[7] = {};
-  for (const auto& s : c.sensors) has[static_cast<int>(s.kind)] = true;
+// Android's calibrated sensor reports). The streams not used are freed.
+SensorStreams toStreams(Collected& c, const std::optional<ClockOffset>& boot, std::vector<std::string>& notes) {
   const auto use = [&](GnssLoggerSensor cal, GnssLoggerSensor uncal) {
-    return has[static_cast<int>(cal)] ? cal : uncal;
+    return c.has[static_cast<int>(cal)] ? cal : uncal;
   };
   const GnssLoggerSensor accel = use(GnssLoggerSensor::kAccel, GnssLoggerSensor::kUncalAccel);
   const GnssLoggerSensor gyro = use(GnssLoggerSensor::kGyro, GnssLoggerSensor::kUncalGyro);
   const GnssLoggerSensor mag = use(GnssLoggerSensor::kMag, GnssLoggerSensor::kUncalMag);
-  if (accel == GnssLoggerSensor::kUncalAccel && has[static_cast<int>(accel)])
+  if (accel == GnssLoggerSensor::kUncalAccel && c.has[static_cast<int>(accel)])
     notes.push_back("accelerometer, gyroscope, magnetometer from the Uncal* lines minus their bias estimates");
   SensorStreams st;
-  for (const GnssLoggerSensorLine& s : c.sensors) {
-    if (!s.elapsed_ns && !s.utc_ms) continue;
-    const std::int64_t t = sensorTime_ns(s, boot);
-    if (s.kind == accel)
-      st.accel_mps2.push_back({t, corrected(s), s.line});
-    else if (s.kind == gyro)
-      st.gyro_radps.push_back({t, corrected(s), s.line});
-    else if (s.kind == mag)
-      st.mag_uT.push_back({t, corrected(s), s.line});
-    else if (s.kind == GnssLoggerSensor::kOrientation)
-      st.attitude.push_back({t, s.value.x, s.value.y, s.value.z, s.line});
+  const auto take = [&](GnssLoggerSensor kind, std::vector<TimedVec3>& to) {
+    const auto k = static_cast<std::size_t>(kind);
+    toUtc(c.vec[k], c.on_boot_clock[k], boot);
+    to = std::move(c.vec[k]);
+  };
+  take(accel, st.accel_mps2);
+  take(gyro, st.gyro_radps);
+  take(mag, st.mag_uT);
+  const auto o = static_cast<std::size_t>(GnssLoggerSensor::kOrientation);
+  toUtc(c.attitude, c.on_boot_clock[o], boot);
+  st.attitude = std::move(c.attitude);
+  for (std::size_t k = 0; k < kKinds; ++k) {
+    std::vector<TimedVec3>().swap(c.vec[k]);
+    std::vector<bool>().swap(c.on_boot_clock[k]);
   }
   return st;
 }
@@ -101,7 +149,7 @@ Recording readGnssLoggerRecording(std::istream& in, const std::string& file, con
   r.format = InputFormat::kGnssLogger;
   Collected c;
   GnssLoggerHandler h;
-  h.on_sensor = [&](const GnssLoggerSensorLine& s) { c.sensors.push_back(s); };
+  h.on_sensor = [&](const GnssLoggerSensorLine& s) { collect(c, s); };
   h.on_fix = [&](const GnssLoggerFix& f) { c.fixes.push_back(f); };
   c.nmea = std::make_unique<NmeaLineReader>(file);
   h.on_nmea = [&](std::string_view line, std::size_t line_no) { c.nmea->addLine(line, line_no); };
@@ -150,8 +198,7 @@ Recording readGnssLoggerRecording(std::istream& in, const std::string& file, con
   sensor_tally.file = file;
   sensor_tally.format = "gnsslogger sensors";
   SensorStreams streams = toStreams(c, boot, r.notes);
-  const std::size_t sensor_lines = c.sensors.size();
-  std::vector<GnssLoggerSensorLine>().swap(c.sensors);  // in the streams now: freed before merging
+  const std::size_t sensor_lines = c.sensor_lines;
   MergedSensors merged = mergeSensorStreams(std::move(streams), file, options.timeline, sensor_tally, r.timeline);
   r.sensors = std::move(merged.series);
   sensor_tally.records = r.sensors.samples.size();
