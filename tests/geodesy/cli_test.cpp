@@ -16,6 +16,7 @@
 #include "geodesy/frame.hpp"
 #include "geodesy/magnetic.hpp"
 #include "independent_geodesy.hpp"
+#include "temp_dir.hpp"
 
 using namespace trenchtrace::geodesy;
 namespace tg = trenchtrace::testgeo;
@@ -211,8 +212,8 @@ TEST(CliCrs, BadLinesNameTheLineAndTheFieldAndTheRestGoesOn) {
 }
 
 TEST(CliCrs, MissingGridSaysHowToGetIt) {
-  const fs::path empty = fs::temp_directory_path() / "trenchtrace_cli_empty_proj";
-  fs::create_directories(empty);
+  const trenchtrace::testing::TempDir dir;  // an empty folder of this test's own
+  const fs::path& empty = dir.path();
   const CliRun r = cli("crs --from gnss --to EPSG:2154+5720", "0.2 48 100 2026.9\n",
                     "PROJ_DATA='" + empty.string() + ":/usr/share/proj' XDG_DATA_HOME='" + empty.string() + "'");
   EXPECT_EQ(r.exit_code, 1);

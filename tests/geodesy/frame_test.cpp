@@ -16,6 +16,7 @@
 
 #include "core/errors.hpp"
 #include "independent_geodesy.hpp"
+#include "temp_dir.hpp"
 
 using trenchtrace::GeodesyError;
 using namespace trenchtrace::geodesy;
@@ -372,8 +373,8 @@ TEST(OutputFrame, DescribeGivesPipelineAndAccuracy) {
 
 TEST(OutputFrame, MissingGridSaysHowToGetIt) {
   namespace fs = std::filesystem;
-  const fs::path empty = fs::temp_directory_path() / "trenchtrace_geo_empty_proj";
-  fs::create_directories(empty);
+  const trenchtrace::testing::TempDir dir;  // an empty folder of this test's own
+  const fs::path& empty = dir.path();
   const char* old_data = std::getenv("PROJ_DATA");
   const std::string saved = old_data ? old_data : "";
   const char* old_xdg = std::getenv("XDG_DATA_HOME");

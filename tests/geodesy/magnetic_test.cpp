@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/errors.hpp"
+#include "temp_dir.hpp"
 
 using trenchtrace::GeodesyError;
 using trenchtrace::InputError;
@@ -48,10 +49,11 @@ std::vector<OfficialRow> readOfficialTable() {
   return rows;
 }
 
+// A file in this test process's own folder, removed at exit (a fixed name under /tmp would be
+// shared with parallel runs and other users).
 std::string writeTemp(const std::string& name, const std::string& content) {
-  const auto path = std::filesystem::temp_directory_path() / ("trenchtrace_geo_" + name);
-  std::ofstream(path) << content;
-  return path.string();
+  static const trenchtrace::testing::TempDir dir;
+  return dir.write(name, content);
 }
 
 std::string cofText() {

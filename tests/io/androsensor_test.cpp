@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/errors.hpp"
+#include "temp_dir.hpp"
 
 using trenchtrace::InputError;
 using trenchtrace::UtcTime;
@@ -391,16 +392,10 @@ TEST(AndroSensor, ClockSetDuringRecordingIsNoted) {
 }
 
 TEST(AndroSensor, ReadsAFileAndRejectsAMissingOne) {
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / "trenchtrace_androsensor_test.csv";
-  {
-    std::ofstream out(path, std::ios::binary);
-    out << kFullHeader << kFullRows;
-  }
-  const AndroSensorData data = readAndroSensorFile(path.string());
-  std::filesystem::remove(path);
+  const trenchtrace::testing::TempDir dir;
+  const std::string path = dir.write("androsensor.csv", kFullHeader + kFullRows);
+  const AndroSensorData data = readAndroSensorFile(path);
   EXPECT_EQ(data.sensors.samples.size(), 3u);
-  EXPECT_EQ(data.sensors.tally.file, path.string());
-  EXPECT_THROW(readAndroSensorFile((std::filesystem::temp_directory_path() / "no_such.csv").string()),
-               InputError);
+  EXPECT_EQ(data.sensors.tally.file, path);
+  EXPECT_THROW(readAndroSensorFile(dir.file("no_such.csv")), InputError);
 }

@@ -1,43 +1,17 @@
 #pragma once
-// Test helpers: a temporary folder removed at the end, small files written into it, and zips made
-// with libzip (deflated, any entry name, so that crafted archives can be tested).
+// Test helpers: a temporary folder removed at the end, small files written into it (TempDir,
+// tests/temp_dir.hpp), and zips made with libzip (deflated, any entry name, so that crafted
+// archives can be tested).
 #include <zip.h>
 
-#include <filesystem>
-#include <fstream>
-#include <random>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "temp_dir.hpp"
+
 namespace trenchtrace::testing {
-
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() / ("trenchtrace-io-" + std::to_string(rd()) + std::to_string(rd()));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::string write(const std::string& name, const std::string& content) const {
-    const auto p = path_ / name;
-    std::filesystem::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << content;
-    return p.string();
-  }
-
- private:
-  std::filesystem::path path_;
-};
 
 // Writes a zip at `path` with the given (name, content) entries, deflated.
 inline void writeZip(const std::string& path, const std::vector<std::pair<std::string, std::string>>& entries) {
