@@ -13,6 +13,10 @@ struct KnownPoint {
   double E_m = 0;
   double N_m = 0;
   double H_m = 0;
+  // The given coordinates' own accuracy (1-sigma per axis), as the surveyor states it; the `best`
+  // method weighs the point's constraint with it.
+  double sigma_xy_m = 0.02;
+  double sigma_H_m = 0.02;
 };
 
 // A static stop of the walk. The same id seen again is the same place.

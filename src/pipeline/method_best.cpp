@@ -308,7 +308,7 @@ MethodOutput runBestMethod(const PreparedSurvey& p, const BestOptions& options) 
   std::vector<estimate::HeightStation> h_stations(w.station_ids.size());
   for (std::size_t s = 0; s < p.stops.size(); ++s) {
     const Station& st = survey.stations[s];
-    if (st.known) h_stations[w.station_of_stop[s]] = {true, st.known->H_m, 0.02};
+    if (st.known) h_stations[w.station_of_stop[s]] = {true, st.known->H_m, st.known->sigma_H_m};
   }
   std::vector<estimate::HeightStop> h_stops;
   double pressure_sum = 0;
@@ -342,7 +342,7 @@ MethodOutput runBestMethod(const PreparedSurvey& p, const BestOptions& options) 
   std::vector<estimate::AdjustmentStation> stations(w.station_ids.size());
   for (std::size_t s = 0; s < p.stops.size(); ++s) {
     const Station& st = survey.stations[s];
-    if (st.known) stations[w.station_of_stop[s]] = {true, st.known->E_m, st.known->N_m, 0.02};
+    if (st.known) stations[w.station_of_stop[s]] = {true, st.known->E_m, st.known->N_m, st.known->sigma_xy_m};
   }
   std::vector<estimate::AdjustmentStop> stops;
   for (std::size_t s = 0; s < p.stops.size(); ++s) stops.push_back({w.station_of_stop[s]});

@@ -94,6 +94,20 @@ TEST(SurveyFile, PhoneHeightAndCalibrationUncertainties) {
             std::string::npos);
 }
 
+TEST(SurveyFile, KnownPointsCarryTheirOwnAccuracy) {
+  Survey survey = io::parseSurvey(kMinimal, "x.json");
+  EXPECT_DOUBLE_EQ(survey.stations[0].known->sigma_xy_m, 0.02);  // defaults: a surveyed point
+  EXPECT_DOUBLE_EQ(survey.stations[0].known->sigma_H_m, 0.02);
+  survey = io::parseSurvey(replaced(kMinimal, "\"H\": 60}", "\"H\": 60, \"sigma_xy_m\": 0.05, \"sigma_H_m\": 0.003}"), "x.json");
+  EXPECT_DOUBLE_EQ(survey.stations[0].known->sigma_xy_m, 0.05);
+  EXPECT_DOUBLE_EQ(survey.stations[0].known->sigma_H_m, 0.003);
+  EXPECT_DOUBLE_EQ(survey.stations[2].known->sigma_H_m, 0.003);  // the same point at its revisit
+  const std::string zero = errorOf(replaced(kMinimal, "\"H\": 60}", "\"H\": 60, \"sigma_H_m\": 0}"));
+  EXPECT_NE(zero.find("'stations[0].known.sigma_H_m'"), std::string::npos) << zero;
+  EXPECT_NE(errorOf(replaced(kMinimal, "\"H\": 60}", "\"H\": 60, \"sigma_xy_m\": \"2 cm\"}")).find("sigma_xy_m"),
+            std::string::npos);
+}
+
 TEST(SurveyFile, InputFormatIsOptionalAndNewFormatsAreAccepted) {
   const Survey s = io::parseSurvey(replaced(kMinimal, ", \"format\": \"nmea\"", ""), "/data/site/survey.json");
   EXPECT_EQ(s.inputs[0].format, "auto");  // detected from the content when read
