@@ -41,6 +41,7 @@ enum class Stream : std::uint64_t {
   Barometer,    // barometer noise and weather random walk
   AccelRandomWalk,
   GyroBiasWalk,
+  ControlPoints,  // the errors of the known points' given coordinates
 };
 
 class RandomStream {

@@ -34,6 +34,9 @@ void checkSpec(const SimulationSpec& spec) {
   if (!(spec.phone.heading.scale > 0)) throw ConfigError("simulation: heading scale must be > 0");
   if (spec.phone.heading.offset_max_deg < spec.phone.heading.offset_min_deg)
     throw ConfigError("simulation: heading offset_max_deg is below offset_min_deg");
+  // The survey reader's range for a known point's stated sigma.
+  for (const double sigma : {spec.control.sigma_xy_m, spec.control.sigma_H_m})
+    if (!(sigma >= 0.0005 && sigma <= 100)) throw ConfigError("simulation: control sigmas must be 0.0005 to 100 m");
   std::set<std::string> ids;
   for (const RouteStation& s : spec.route.stations)
     if (!ids.insert(s.id).second) throw ConfigError("simulation: station '" + s.id + "' defined twice");
@@ -235,12 +238,17 @@ void writeSurveyJson(const SimulationSpec& spec, const WrittenCalibration& calib
   j["inputs"] = nlohmann::ordered_json::array(
       {{{"path", "gnss.nmea"}, {"format", "nmea"}}, {{"path", "sensors.csv"}, {"format", "androsensor"}}});
   auto stations = nlohmann::ordered_json::array();
+  const std::map<std::string, ControlError> control_error = drawControlErrors(spec.route, spec.control, spec.seed);
   std::set<std::string> written;  // a known point's coordinates once, on its first stop
   for (const std::string& id : spec.route.visits) {
     nlohmann::ordered_json s = {{"id", id}};
     const RouteStation& st = spec.route.station(id);
-    if (st.known && written.insert(id).second)
-      s["known"] = {{"E", st.E_m}, {"N", st.N_m}, {"H", st.H_m}};
+    if (st.known && written.insert(id).second) {
+      const ControlError& d = control_error.at(id);
+      auto mm = [](double v_m) { return std::round(v_m * 1000.0) / 1000.0; };  // as a surveyor gives them
+      s["known"] = {{"E", mm(st.E_m + d.E_m)}, {"N", mm(st.N_m + d.N_m)}, {"H", mm(st.H_m + d.H_m)},
+                    {"sigma_xy_m", spec.control.sigma_xy_m}, {"sigma_H_m", spec.control.sigma_H_m}};
+    }
     stations.push_back(s);
   }
   j["stations"] = stations;
@@ -287,6 +295,21 @@ WrittenCalibration drawCalibration(const CalibrationSpec& spec, const PhoneTruth
   const double step_factor = 1.0 + on * (spec.step_model_error + e_step);
   c.step_model = {walker.a * step_factor, walker.d_m * step_factor};
   return c;
+}
+
+std::map<std::string, ControlError> drawControlErrors(const Route& route, const ControlSpec& spec,
+                                                     std::uint64_t seed) {
+  // Three draws per known station in route order whatever `perfect` says, so that switching it
+  // leaves every other error as it was.
+  RandomStream rng(seed, Stream::ControlPoints);
+  const double on = spec.perfect ? 0.0 : 1.0;
+  std::map<std::string, ControlError> out;
+  for (const RouteStation& st : route.stations) {
+    if (!st.known) continue;
+    const double dE = rng.normal(spec.sigma_xy_m), dN = rng.normal(spec.sigma_xy_m), dH = rng.normal(spec.sigma_H_m);
+    out[st.id] = {on * dE, on * dN, on * dH};
+  }
+  return out;
 }
 
 SimulationOutput simulateSurvey(const SimulationSpec& spec, const std::string& out_dir) {

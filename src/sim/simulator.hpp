@@ -4,6 +4,7 @@
 // from SimulationSpec::seed (std::mt19937_64 streams): same spec, same bytes.
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,14 @@ struct CalibrationSpec {
   double step_model_error = 0;            // relative
 };
 
+// The known points' given coordinates: a surveyor's, with their own error. `perfect` writes the
+// true coordinates; the stated sigmas are written into survey.json either way.
+struct ControlSpec {
+  bool perfect = false;
+  double sigma_xy_m = 0.02;  // 1-sigma per axis, east and north
+  double sigma_H_m = 0.02;
+};
+
 // The calibration survey.json carries.
 struct WrittenCalibration {
   double heading_scale = 1;
@@ -38,6 +47,13 @@ struct WrittenCalibration {
 };
 WrittenCalibration drawCalibration(const CalibrationSpec& spec, const PhoneTruth& phone, const StepModel& walker,
                                    std::uint64_t seed);
+
+// The error of each known station's given coordinates (by id), drawn from the seed.
+struct ControlError {
+  double E_m = 0, N_m = 0, H_m = 0;
+};
+std::map<std::string, ControlError> drawControlErrors(const Route& route, const ControlSpec& spec,
+                                                     std::uint64_t seed);
 
 struct SimulationSpec {
   std::string name = "simulated survey";
@@ -53,6 +69,7 @@ struct SimulationSpec {
   double gnss_hdop = 0.9;
   bool gnss_gst = true;      // write $GPGST (the receiver's sigmas); Android phones often do not
   CalibrationSpec calibration;
+  ControlSpec control;
   geodesy::FrameOptions frame;  // Lambert 93 + NGF-IGN69 (RAF20) by default
   // WMM .COF file; empty: MagneticModel::findDefault(), and survey.json carries no path.
   std::string magnetic_model_path;

@@ -98,6 +98,8 @@ std::vector<Field> specFields(SimulationSpec& s) {
       {"calibration.heading_scale_error", &c.heading_scale_error},
       {"calibration.heading_offset_error_deg", &c.heading_offset_error_deg},
       {"calibration.step_model_error", &c.step_model_error},
+      {"control.perfect", &s.control.perfect}, {"control.sigma_xy_m", &s.control.sigma_xy_m},
+      {"control.sigma_H_m", &s.control.sigma_H_m},
   };
 }
 
@@ -334,7 +336,7 @@ SimulationSpec simulationSpecFromJson(const std::string& json_text, const std::s
     for (const auto& [key, value] : root.items()) {
       static const std::vector<std::string> top = {"scenario", "profile", "name", "seed", "start_utc", "crs",
                                                    "vertical_crs", "geoid_grid", "magnetic_model", "stations",
-                                                   "visits", "walker", "timeline", "phone", "gnss", "calibration"};
+                                                   "visits", "walker", "timeline", "phone", "gnss", "calibration", "control"};
       if (std::find(top.begin(), top.end(), key) == top.end()) probe.fail(key, "unknown key");
     }
     if (root.contains("scenario")) {
@@ -363,7 +365,7 @@ SimulationSpec simulationSpecFromJson(const std::string& json_text, const std::s
   if (root.contains("magnetic_model")) spec.magnetic_model_path = resolve(r.text(root, "magnetic_model"), base_dir);
   readStations(root, spec, r);
   readVisits(root, spec, r);
-  for (const char* s : {"walker", "timeline", "phone", "gnss", "calibration"})
+  for (const char* s : {"walker", "timeline", "phone", "gnss", "calibration", "control"})
     if (root.contains(s)) r.section(root.at(s), s);
   return spec;
 }

@@ -44,7 +44,12 @@ TEST(BestMethod, BeatsTheThesisMethodAndItsBoundsHold) {
   const fs::path dir = fs::temp_directory_path() / ("trenchtrace-best-" + std::to_string(getpid()));
   MethodErrors best, thesis;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    const auto out = sim::simulateSurvey(sim::thesisScenario(seed), dir.string());
+    // P0's given coordinates exact: with 6 runs, its 2 cm error (common to every epoch of a run)
+    // would make the Z coverage a draw of 6. The 200-run coverage with those errors is
+    // bench/results/accuracy.md; tests/pipeline/nees_test.cpp keeps them.
+    sim::SimulationSpec spec = sim::thesisScenario(seed);
+    spec.control.perfect = true;
+    const auto out = sim::simulateSurvey(spec, dir.string());
     const Survey survey = io::readSurveyFile(out.survey_json);
     const auto prepared = pipeline::prepareSurvey(survey);
     const auto truth = sim::readTruthCsv(out.truth_csv);

@@ -99,9 +99,13 @@ TEST_F(RoundTrip, SurveyReaderAcceptsTheSurveyFile) {
   const char* ids[] = {"P0", "P1", "P2", "P1", "P0"};
   for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(s.stations[i].id, ids[i]);
   ASSERT_TRUE(s.stations[0].known.has_value());
-  EXPECT_DOUBLE_EQ(s.stations[0].known->E_m, 491000.0);
-  EXPECT_DOUBLE_EQ(s.stations[0].known->N_m, 6770000.0);
-  EXPECT_DOUBLE_EQ(s.stations[0].known->H_m, 60.0);
+  // The given coordinates: the truth plus the surveyor's error the simulator drew (2 cm).
+  EXPECT_NEAR(s.stations[0].known->E_m, 491000.0, 0.1);
+  EXPECT_NEAR(s.stations[0].known->N_m, 6770000.0, 0.1);
+  EXPECT_NEAR(s.stations[0].known->H_m, 60.0, 0.1);
+  EXPECT_NE(s.stations[0].known->H_m, 60.0);
+  EXPECT_DOUBLE_EQ(s.stations[0].known->sigma_xy_m, 0.02);
+  EXPECT_DOUBLE_EQ(s.stations[0].known->sigma_H_m, 0.02);
 }
 
 }  // namespace

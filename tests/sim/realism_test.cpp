@@ -11,6 +11,8 @@
 #include <numbers>
 #include <regex>
 
+#include <nlohmann/json.hpp>
+
 #include "core/errors.hpp"
 #include "sim/random.hpp"
 #include "sim/sensor_model.hpp"
@@ -178,6 +180,41 @@ TEST(Profile, CalibrationErrorsHaveTheConfiguredSpread) {
   EXPECT_EQ(c.heading_scale, phone.heading_scale);
   EXPECT_EQ(c.heading_offset_deg, phone.heading_offset_deg);
   EXPECT_EQ(c.step_model.a, walker.a);
+}
+
+TEST(Control, KnownPointErrorsHaveTheConfiguredSpreadAndReachSurveyJson) {
+  ControlSpec spec;
+  spec.sigma_xy_m = 0.02, spec.sigma_H_m = 0.05;
+  Route route;
+  route.stations = {{"A", 0, 0, 0, true}, {"B", 10, 0, 0, false}, {"C", 20, 0, 0, true}};
+  double s_E = 0, s_N = 0, s_H = 0, s_AC = 0;
+  const int n = 2000;
+  for (int seed = 1; seed <= n; ++seed) {
+    const auto e = drawControlErrors(route, spec, static_cast<std::uint64_t>(seed));
+    ASSERT_EQ(e.size(), 2u);  // the known stations only
+    s_E += std::pow(e.at("A").E_m, 2), s_N += std::pow(e.at("C").N_m, 2), s_H += std::pow(e.at("A").H_m, 2);
+    s_AC += e.at("A").E_m * e.at("C").E_m;  // independent points
+  }
+  EXPECT_NEAR(std::sqrt(s_E / n) / spec.sigma_xy_m, 1.0, 0.06);
+  EXPECT_NEAR(std::sqrt(s_N / n) / spec.sigma_xy_m, 1.0, 0.06);
+  EXPECT_NEAR(std::sqrt(s_H / n) / spec.sigma_H_m, 1.0, 0.06);
+  EXPECT_LT(std::abs(s_AC / n) / (spec.sigma_xy_m * spec.sigma_xy_m), 0.1);
+  ControlSpec perfect = spec;
+  perfect.perfect = true;
+  EXPECT_EQ(drawControlErrors(route, perfect, 3).at("C").H_m, 0.0);
+
+  // The survey file carries the drawn coordinates and the stated sigmas.
+  SimulationSpec sim = testing::thesisSpec(4);
+  sim.control = spec;
+  const testing::TempDir dir("control_errors");
+  const auto out = simulateSurvey(sim, dir);
+  const auto j = nlohmann::json::parse(testing::readText(out.survey_json));
+  const auto e = drawControlErrors(sim.route, spec, 4).at("P0");
+  const auto& known = j["stations"][0]["known"];
+  EXPECT_NEAR(known["E"].get<double>(), sim.route.station("P0").E_m + e.E_m, 0.0005);  // written in mm
+  EXPECT_NEAR(known["H"].get<double>(), sim.route.station("P0").H_m + e.H_m, 0.0005);
+  EXPECT_GT(std::abs(e.H_m), 1e-6);
+  EXPECT_DOUBLE_EQ(known["sigma_H_m"].get<double>(), 0.05);
 }
 
 TEST(Profile, BarometerDriftsWithTheWeatherAndHasItsNoise) {

@@ -51,6 +51,8 @@ TEST(SurveyJson, CarriesExactlyTheProductsKeys) {
   spec.calibration.heading_scale_sigma = spec.calibration.heading_offset_sigma_deg = 0;
   spec.calibration.step_model_sigma = 0;
   spec.calibration.heading_offset_error_deg = 0.25;
+  spec.control.perfect = true;  // the true coordinates, with the stated sigmas
+  spec.control.sigma_H_m = 0.005;
   const testing::TempDir dir_survey_json("survey_json");
   const auto out = simulateSurvey(spec, dir_survey_json);
   const auto j = nlohmann::json::parse(testing::readText(out.survey_json));
@@ -70,7 +72,7 @@ TEST(SurveyJson, CarriesExactlyTheProductsKeys) {
   EXPECT_EQ(j["inputs"], nlohmann::json::parse(R"([{"path": "gnss.nmea", "format": "nmea"},
                                                    {"path": "sensors.csv", "format": "androsensor"}])"));
   EXPECT_EQ(j["stations"], nlohmann::json::parse(R"([
-      {"id": "P0", "known": {"E": 491000.0, "N": 6770000.0, "H": 60.0}},
+      {"id": "P0", "known": {"E": 491000.0, "N": 6770000.0, "H": 60.0, "sigma_xy_m": 0.02, "sigma_H_m": 0.005}},
       {"id": "P1"}, {"id": "P2"}, {"id": "P1"}, {"id": "P0"}])"));
 }
 
