@@ -27,7 +27,11 @@ struct HeightErrorModel {
 struct BestOptions {
   WalkErrorModel walk;
   HeightErrorModel height;
-  double gnss_correlation_time_s = 60.0;  // of the phone GNSS errors (Gauss-Markov, whitened)
+  // Of the phone GNSS errors (Gauss-Markov, whitened). Shorter than the simulated wander's 120 s:
+  // the satellite-set jumps, the settling and the walking/static change of sigma decorrelate the
+  // errors faster than one Gauss-Markov process; 40 s gave the smallest errors and honest bounds
+  // in a sweep (docs/method-best.md, "GNSS correlation time").
+  double gnss_correlation_time_s = 40.0;
   double gnss_sigma_floor_m = 1.5;        // reported accuracies are never trusted below this
 };
 
