@@ -3,7 +3,9 @@
 #include <stdlib.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 
 #include "core/errors.hpp"
 #include "io/survey_file.hpp"
@@ -51,12 +53,42 @@ double Prediction::worstStationBound95Xy_m() const {
   return worst;
 }
 
+double informationEquivalentReportFactor(const sim::GnssErrorSpec& gnss, double floor_m) {
+  const double w = std::clamp(gnss.reported_error_weight, 0.0, 1.0), s = std::max(gnss.reported_scatter, 0.0);
+  const double sigma_m = gnss.reported_sigma_factor * gnss.motion_factor *
+                         std::hypot(gnss.sigma_horizontal_m, gnss.white_horizontal_m);
+  if (!(sigma_m > 0)) return 1.0;
+  // E[1 / max(r, floor)²] over ρ ~ Rayleigh(1) (the error's length in per-axis sigmas) and
+  // x ~ N(0, s), by the midpoint rule on [0, 12] × [-6s, 6s]: smooth integrands, 0.1 % is plenty.
+  constexpr int kRho = 2400, kX = 121;
+  const double c = std::sqrt(std::numbers::pi / 2.0), d_rho = 12.0 / kRho;
+  double info = 0, weight_sum = 0;
+  for (int i = 0; i < kRho; ++i) {
+    const double rho = (i + 0.5) * d_rho, p_rho = rho * std::exp(-0.5 * rho * rho) * d_rho;
+    for (int k = 0; k < kX; ++k) {
+      const double x = s > 0 ? s * (-6.0 + 12.0 * (k + 0.5) / kX) : 0.0;
+      const double p_x = s > 0 ? std::exp(-0.5 * (x / s) * (x / s)) : (k == 0 ? 1.0 : 0.0);
+      const double r = std::max(sigma_m * ((1 - w) + w * rho / c) * std::exp(x), floor_m);
+      info += p_rho * p_x / (r * r);
+      weight_sum += p_rho * p_x;
+    }
+  }
+  const double r_equivalent = 1.0 / std::sqrt(info / weight_sum);
+  return std::max(r_equivalent, floor_m) / sigma_m;
+}
+
 sim::SimulationSpec withoutRandomErrors(sim::SimulationSpec spec) {
   spec.phone.noise = false;
   spec.walker.variation = false;
   spec.walker.wobble = false;
   spec.gnss.enabled = false;
-  spec.gnss.reported_scatter = 0;  // the receiver reports its model's sigma
+  // The receiver reports a sigma that follows its actual error and scatters; the adjustment weighs
+  // each fix with it. What the GNSS then brings is the mean of 1/sigma² over those reports, more
+  // than 1/(mean sigma)²: without errors, report the sigma that carries that same information.
+  spec.gnss.reported_sigma_factor *=
+      informationEquivalentReportFactor(spec.gnss, pipeline::BestOptions{}.gnss_sigma_floor_m);
+  spec.gnss.reported_scatter = 0;
+  spec.control.perfect = true;      // the known points' stated sigmas stay
   // The calibration's errors stay drawn (they move the estimate, not its covariance); its stated
   // sigmas are what the adjustment weighs the priors with.
   return spec;

@@ -49,6 +49,13 @@ struct Prediction {
   double worstStationBound95Xy_m() const;
 };
 
+// The factor on the receiver's reported sigma that, with the errors off (the report then is the
+// model's sigma, here taken while walking), gives the adjustment the same mean GNSS information
+// 1/max(report, floor)² as the scattered reports of a run with errors (GnssErrorSpec: a report
+// pulled towards the epoch's own error by reported_error_weight, times exp(N(0, reported_scatter))).
+// 1 for a receiver that reports its model's sigma; < 1 for scattered reports.
+double informationEquivalentReportFactor(const sim::GnssErrorSpec& gnss, double floor_m);
+
 // The spec with every random error switched off (what predictSurvey simulates).
 sim::SimulationSpec withoutRandomErrors(sim::SimulationSpec spec);
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <random>
 
 #include "io/survey_file.hpp"
 #include "pipeline/method_best.hpp"
@@ -55,6 +56,37 @@ double monteCarloP95(const std::string& scenario, std::uint64_t first_seed, int 
 }
 
 }  // namespace
+
+TEST(InformationEquivalentReport, MatchesSampledReportsOfTheSimulatedReceiver) {
+  sim::GnssErrorSpec gnss;  // the thesis phone: reports pulled half-way to the error, scattered 0.25
+  const double sigma_m = gnss.motion_factor * std::hypot(gnss.sigma_horizontal_m, gnss.white_horizontal_m);
+  // The same reports drawn (own generator): the mean information 1/max(r, floor)².
+  auto sampled = [&](const sim::GnssErrorSpec& g, double floor_m) {
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> n01(0, 1);
+    double info = 0;
+    const int n = 400000;
+    for (int i = 0; i < n; ++i) {
+      const double e = std::hypot(sigma_m * n01(rng), sigma_m * n01(rng)) / std::sqrt(M_PI / 2);
+      const double r = ((1 - g.reported_error_weight) * sigma_m + g.reported_error_weight * e) *
+                       std::exp(g.reported_scatter * n01(rng));
+      info += 1 / std::pow(std::max(r, floor_m), 2);
+    }
+    return std::max(1 / std::sqrt(info / n), floor_m) / sigma_m;
+  };
+  const double f = plan::informationEquivalentReportFactor(gnss, 1.5);
+  EXPECT_NEAR(f, sampled(gnss, 1.5), 0.005);
+  EXPECT_LT(f, 0.9);  // scattered reports carry more information than their mean says
+  // Exact cases: a receiver that reports its model's sigma; log-normal scatter alone, e^(-s²).
+  sim::GnssErrorSpec exact = gnss;
+  exact.reported_error_weight = 0, exact.reported_scatter = 0;
+  EXPECT_NEAR(plan::informationEquivalentReportFactor(exact, 0.1), 1.0, 1e-9);
+  exact.reported_scatter = 0.3;
+  EXPECT_NEAR(plan::informationEquivalentReportFactor(exact, 0.1), std::exp(-0.09), 1e-3);
+  // A floor above every report: the adjustment sees the floor.
+  EXPECT_NEAR(plan::informationEquivalentReportFactor(gnss, 1000), 1000 / sigma_m, 1e-9);
+  EXPECT_NEAR(plan::informationEquivalentReportFactor(gnss, 3.0), sampled(gnss, 3.0), 0.005);
+}
 
 TEST_F(Prediction, OneKnownPointIsNotClassAFarFromIt) {
   const plan::Prediction p = plan::predictSurvey(plan::planFromScenario("thesis").spec);
