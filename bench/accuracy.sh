@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The accuracy benchmark: every scenario x every method, Monte-Carlo over seeds, on both cores.
-# Usage: bash bench/accuracy.sh [SEEDS]   (default 50)  -> bench/results/accuracy.md
+# Usage: bash bench/accuracy.sh [SEEDS]   (default 200)  -> bench/results/accuracy.md
 # BUILD_DIR selects the build folder (default: build).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-seeds="${1:-50}"
+seeds="${1:-200}"
 build="${BUILD_DIR:-build}"
 shared="$(cd .. && pwd)/shared"
 export PROJ_DATA="$shared/data/proj:/usr/share/proj"
