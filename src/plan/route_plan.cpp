@@ -50,7 +50,7 @@ class Reader {
 };
 
 // The keys of a plan file made of legs (docs/plan.md).
-const std::set<std::string> kLegPlanKeys = {"name", "start", "crs", "legs", "traverse", "known_points", "calibration",
+const std::set<std::string> kLegPlanKeys = {"name", "start", "crs", "legs", "traverse", "known_points", "known_point_accuracy", "calibration",
                                             "profile", "magnetic_model", "flexible_network", "advice", "description"};
 // The keys a plan adds to a simulator spec.
 const std::set<std::string> kPlanOnlyKeys = {"flexible_network", "advice", "description"};
@@ -187,6 +187,19 @@ PlanRequest fromLegs(const json& root, const Reader& r, const std::string& base_
       r.fail("calibration.sigma_heading_scale", "must be in (0, 0.2] (a fraction: 0.005 is 0.5 %)");
     if (cs.step_model_sigma <= 0 || cs.step_model_sigma > 0.2)
       r.fail("calibration.sigma_step_scale", "must be in (0, 0.2] (a fraction: 0.01 is 1 %)");
+  }
+  if (root.contains("known_point_accuracy")) {
+    const json& k = root.at("known_point_accuracy");
+    if (!k.is_object()) r.fail("known_point_accuracy", "must be an object");
+    for (const auto& [key, value] : k.items())
+      if (key != "sigma_xy_m" && key != "sigma_H_m")
+        r.fail("known_point_accuracy." + key, "unknown key (known: sigma_xy_m, sigma_H_m)");
+    sim::ControlSpec& cs = spec.control;
+    cs.sigma_xy_m = r.number(k, "sigma_xy_m", "known_point_accuracy.", cs.sigma_xy_m);
+    cs.sigma_H_m = r.number(k, "sigma_H_m", "known_point_accuracy.", cs.sigma_H_m);
+    for (auto [key, value] : {std::pair{"sigma_xy_m", cs.sigma_xy_m}, std::pair{"sigma_H_m", cs.sigma_H_m}})
+      if (!(value >= 0.0005 && value <= 100))
+        r.fail(std::string("known_point_accuracy.") + key, "must be a 1-sigma between 0.0005 and 100 m");
   }
   readPlanOptions(root, r, plan);
   return plan;

@@ -88,6 +88,18 @@ TEST(InformationEquivalentReport, MatchesSampledReportsOfTheSimulatedReceiver) {
   EXPECT_NEAR(plan::informationEquivalentReportFactor(gnss, 3.0), sampled(gnss, 3.0), 0.005);
 }
 
+TEST_F(Prediction, AKnownPointsStatedAccuracyIsInTheHeightsBounds) {
+  sim::SimulationSpec levelled = sim::namedScenario("thesis", 1), read_off_a_plan = levelled;
+  levelled.control.sigma_H_m = 0.002;
+  read_off_a_plan.control.sigma_H_m = 0.10;
+  const plan::Prediction a = plan::predictSurvey(levelled), b = plan::predictSurvey(read_off_a_plan);
+  // Every station's height is tied to P0's alone: P0's variance adds to P2's (bounds of 1.96 σ).
+  const double added_m2 = std::pow(station(b, "P2").bound95_z_m / 1.96, 2) - std::pow(station(a, "P2").bound95_z_m / 1.96, 2);
+  EXPECT_NEAR(added_m2, 0.10 * 0.10 - 0.002 * 0.002, 0.0005);
+  EXPECT_LT(a.p95_z_m, b.p95_z_m - 0.1);
+  EXPECT_NEAR(a.p95_xy_m, b.p95_xy_m, 0.01);  // heights only
+}
+
 TEST_F(Prediction, OneKnownPointIsNotClassAFarFromIt) {
   const plan::Prediction p = plan::predictSurvey(plan::planFromScenario("thesis").spec);
   ASSERT_EQ(p.stations.size(), 3u);

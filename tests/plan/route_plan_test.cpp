@@ -42,6 +42,7 @@ TEST(RoutePlan, OutAndBackLegsBecomeStationsAndVisits) {
   EXPECT_DOUBLE_EQ(p.spec.calibration.heading_offset_sigma_deg, 0.3);
   EXPECT_DOUBLE_EQ(p.spec.calibration.step_model_sigma, 0.02);
   EXPECT_DOUBLE_EQ(p.spec.calibration.heading_scale_sigma, 0.005);  // the default kept
+  EXPECT_DOUBLE_EQ(p.spec.control.sigma_xy_m, 0.02);                 // the known points' default
   EXPECT_EQ(p.max_added_known_points, 3);
 }
 
@@ -91,5 +92,15 @@ TEST(RoutePlan, BadPlansNameTheFileAndTheField) {
             "street.plan.json: field 'calibration.sigma_step_scale': must be in (0, 0.2] (a fraction: 0.01 is 1 %)");
   EXPECT_EQ(errorOf(R"({"legs": [{"length_m": 20, "azimuth_deg": 0}], "advice": {"max_known_points": 1.5}})"),
             "street.plan.json: field 'advice.max_known_points': must be a whole number from 0 to 20");
+  EXPECT_EQ(errorOf(R"({"legs": [{"length_m": 20, "azimuth_deg": 0}], "known_point_accuracy": {"sigma_H_m": 0}})"),
+            "street.plan.json: field 'known_point_accuracy.sigma_H_m': must be a 1-sigma between 0.0005 and 100 m");
   EXPECT_NE(errorOf("{not json").find("street.plan.json: not valid JSON"), std::string::npos);
+}
+
+TEST(RoutePlan, KnownPointAccuracyReachesTheSimulatedSurvey) {
+  const plan::PlanRequest p = plan::planFromJson(
+      R"({"legs": [{"length_m": 20, "azimuth_deg": 0}], "known_point_accuracy": {"sigma_xy_m": 0.01, "sigma_H_m": 0.003}})",
+      "x.plan.json", ".");
+  EXPECT_DOUBLE_EQ(p.spec.control.sigma_xy_m, 0.01);
+  EXPECT_DOUBLE_EQ(p.spec.control.sigma_H_m, 0.003);
 }
