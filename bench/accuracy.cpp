@@ -8,7 +8,6 @@
 // Run through bench/accuracy.sh (sets PROJ_DATA and the WMM file). A method that throws on a run
 // is counted as failed on that run; a survey that cannot be prepared counts for every method.
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,14 +16,13 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <mutex>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <unistd.h>
 
+#include "monte_carlo.hpp"
 #include "provenance.hpp"
 #include "core/dtdict_class.hpp"
 #include "core/errors.hpp"
@@ -39,15 +37,6 @@ namespace fs = std::filesystem;
 using namespace trenchtrace;
 
 namespace {
-
-struct Options {
-  int seeds = 50;
-  int threads = 2;
-  std::vector<std::string> scenarios = sim::scenarioNames();
-  std::string out = "bench/results/accuracy.md";
-  std::string command;
-  bool list = false;  // print the methods and scenarios the table will have, and stop
-};
 
 // What one method did on one scenario over all seeds.
 struct Tally {
@@ -131,10 +120,7 @@ std::map<std::string, Tally> runJob(const std::string& scenario, int seed, const
     for (const auto& m : methods) ++tallies[m].runs_failed, ++tallies[m].failure_reasons["prepare: " + shortReason(why)];
   };
   try {
-    // Each scenario its own seeds (1001.., 2001.., ...): runs of different scenarios are independent.
-    const auto& names = sim::scenarioNames();
-    const auto index = static_cast<std::uint64_t>(std::find(names.begin(), names.end(), scenario) - names.begin());
-    sim::SimulationSpec spec = sim::namedScenario(scenario, 1000 * (index + 1) + static_cast<std::uint64_t>(seed));
+    sim::SimulationSpec spec = sim::namedScenario(scenario, bench::monteCarloSeed(scenario, seed));
     if (const char* wmm = std::getenv("TRENCHTRACE_WMM_COF")) spec.magnetic_model_path = wmm;
     const sim::SimulationOutput sim_out = sim::simulateSurvey(spec, dir.string());
     const Survey survey = io::readSurveyFile(sim_out.survey_json);
@@ -185,30 +171,6 @@ std::string row(const std::string& method, const Tally& t) {
          falseClaims(t.false_a_z, t.claimed_a_z) + " |\n";
 }
 
-Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw ConfigError(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--seeds") o.seeds = std::stoi(value());
-    else if (a == "--threads") o.threads = std::max(1, std::stoi(value()));
-    else if (a == "--out") o.out = value();
-    else if (a == "--command") o.command = value();
-    else if (a == "--list") o.list = true;
-    else if (a == "--scenarios") {
-      o.scenarios.clear();
-      std::stringstream ss(value());
-      for (std::string s; std::getline(ss, s, ',');) o.scenarios.push_back(s);
-    } else throw ConfigError("unknown argument " + a);
-  }
-  for (const auto& s : o.scenarios) sim::namedScenario(s, 1);  // unknown names fail early
-  if (o.command.empty()) o.command = "bench_accuracy --seeds " + std::to_string(o.seeds);
-  return o;
-}
-
 struct ThesisFigures {
   double p95 = 0, max = 0, p50 = 0;
   bool have = false;
@@ -217,9 +179,10 @@ struct ThesisFigures {
 }  // namespace
 
 int main(int argc, char** argv) {
-  Options opt;
+  bench::MonteCarloOptions opt;
   try {
-    opt = parse(argc, argv);
+    // --list: print the methods and scenarios the table will have, and stop.
+    opt = bench::parseMonteCarloOptions(argc, argv, "bench_accuracy", "bench/results/accuracy.md", true);
   } catch (const std::exception& e) {
     std::cerr << "bench_accuracy: " << e.what() << "\n";
     return 2;
@@ -231,30 +194,13 @@ int main(int argc, char** argv) {
     return 0;
   }
   const fs::path work = fs::temp_directory_path() / ("trenchtrace-accuracy-" + std::to_string(getpid()));
-  struct Job {
-    std::string scenario;
-    int seed;
-  };
-  std::vector<Job> jobs;
-  for (const auto& s : opt.scenarios)
-    for (int seed = 1; seed <= opt.seeds; ++seed) jobs.push_back({s, seed});
-
   std::map<std::string, std::map<std::string, Tally>> results;  // scenario -> method -> tally
-  std::mutex mutex;
-  std::atomic<std::size_t> next{0}, done{0};
   const auto t_start = std::chrono::steady_clock::now();
-  const auto worker = [&] {
-    for (std::size_t j; (j = next++) < jobs.size();) {
-      auto tallies = runJob(jobs[j].scenario, jobs[j].seed, work, methods);
-      std::lock_guard<std::mutex> lock(mutex);
-      for (auto& [m, t] : tallies) results[jobs[j].scenario][m].merge(t);
-      std::cerr << "\r" << ++done << "/" << jobs.size() << " surveys" << std::flush;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 0; i < opt.threads; ++i) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  std::cerr << "\n";
+  bench::runEverySurvey(
+      opt, [&](const std::string& scenario, int seed) { return runJob(scenario, seed, work, methods); },
+      [&](const std::string& scenario, std::map<std::string, Tally>& tallies) {
+        for (auto& [m, t] : tallies) results[scenario][m].merge(t);
+      });
   std::error_code ec;
   fs::remove_all(work, ec);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
@@ -336,7 +282,7 @@ int main(int argc, char** argv) {
      << "- machine: " << bench_support::machineSummary() << "\n";
   char buf[128];
   std::snprintf(buf, sizeof buf, "- run time: %.0f s on %d threads (%zu surveys, %zu methods)\n", seconds, opt.threads,
-                jobs.size(), methods.size());
+                opt.scenarios.size() * static_cast<std::size_t>(opt.seeds), methods.size());
   md << buf;
   std::ofstream(opt.out) << md.str();
   std::cout << md.str();

@@ -6,7 +6,6 @@
 //
 // Run through bench/plan.sh (sets PROJ_DATA and the WMM file).
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,13 +14,12 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <mutex>
 #include <sstream>
 #include <random>
-#include <thread>
 
 #include <unistd.h>
 
+#include "monte_carlo.hpp"
 #include "provenance.hpp"
 #include "core/dtdict_class.hpp"
 #include "core/errors.hpp"
@@ -37,14 +35,6 @@ using namespace trenchtrace;
 
 namespace {
 
-struct Options {
-  int seeds = 50;
-  int threads = 2;
-  std::vector<std::string> scenarios = sim::scenarioNames();
-  std::string out = "bench/results/plan.md";
-  std::string command;
-};
-
 struct MonteCarlo {
   int runs = 0, failed = 0;
   std::vector<double> horizontal, vertical;
@@ -58,18 +48,11 @@ sim::SimulationSpec scenarioSpec(const std::string& name, std::uint64_t seed) {
   return spec;
 }
 
-// The accuracy benchmark's seeds: 1000·k + seed for the k-th scenario (bench/accuracy.cpp).
-std::uint64_t monteCarloSeed(const std::string& scenario, int seed) {
-  const auto& names = sim::scenarioNames();
-  const auto k = static_cast<std::uint64_t>(std::find(names.begin(), names.end(), scenario) - names.begin());
-  return 1000 * (k + 1) + static_cast<std::uint64_t>(seed);
-}
-
 MonteCarlo runOne(const std::string& scenario, int seed, const fs::path& work) {
   MonteCarlo mc;
   const fs::path dir = work / (scenario + "-" + std::to_string(seed));
   try {
-    const sim::SimulationOutput run = sim::simulateSurvey(scenarioSpec(scenario, monteCarloSeed(scenario, seed)), dir.string());
+    const sim::SimulationOutput run = sim::simulateSurvey(scenarioSpec(scenario, bench::monteCarloSeed(scenario, seed)), dir.string());
     const Survey survey = io::readSurveyFile(run.survey_json);
     const auto truth = sim::readTruthCsv(run.truth_csv);
     const pipeline::PreparedSurvey prepared = pipeline::prepareSurvey(survey);
@@ -131,29 +114,6 @@ std::pair<double, double> bootstrapP95(const std::vector<std::vector<double>>& r
 }
 
 
-Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw ConfigError(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--seeds") o.seeds = std::stoi(value());
-    else if (a == "--threads") o.threads = std::max(1, std::stoi(value()));
-    else if (a == "--out") o.out = value();
-    else if (a == "--command") o.command = value();
-    else if (a == "--scenarios") {
-      o.scenarios.clear();
-      std::stringstream ss(value());
-      for (std::string s; std::getline(ss, s, ',');) o.scenarios.push_back(s);
-    } else throw ConfigError("unknown argument " + a);
-  }
-  for (const auto& s : o.scenarios) sim::namedScenario(s, 1);
-  if (o.command.empty()) o.command = "bench_plan --seeds " + std::to_string(o.seeds);
-  return o;
-}
-
 std::string cell(double predicted, double simulated) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "%.2f | %.2f | %+.0f %%", predicted, simulated,
@@ -170,9 +130,9 @@ std::string share(double x) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  Options opt;
+  bench::MonteCarloOptions opt;
   try {
-    opt = parse(argc, argv);
+    opt = bench::parseMonteCarloOptions(argc, argv, "bench_plan", "bench/results/plan.md");
   } catch (const std::exception& e) {
     std::cerr << "bench_plan: " << e.what() << "\n";
     return 2;
@@ -187,24 +147,10 @@ int main(int argc, char** argv) {
   }
 
   const fs::path work = fs::temp_directory_path() / ("trenchtrace-plan-bench-" + std::to_string(getpid()));
-  std::vector<std::pair<std::string, int>> jobs;
-  for (const auto& s : opt.scenarios)
-    for (int seed = 1; seed <= opt.seeds; ++seed) jobs.emplace_back(s, seed);
   std::map<std::string, MonteCarlo> simulated;
-  std::mutex mutex;
-  std::atomic<std::size_t> next{0}, done{0};
-  const auto worker = [&] {
-    for (std::size_t j; (j = next++) < jobs.size();) {
-      const MonteCarlo mc = runOne(jobs[j].first, jobs[j].second, work);
-      std::lock_guard<std::mutex> lock(mutex);
-      merge(simulated[jobs[j].first], mc);
-      std::cerr << "\r" << ++done << "/" << jobs.size() << " surveys" << std::flush;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 0; i < opt.threads; ++i) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  std::cerr << "\n";
+  bench::runEverySurvey(
+      opt, [&](const std::string& scenario, int seed) { return runOne(scenario, seed, work); },
+      [&](const std::string& scenario, const MonteCarlo& mc) { merge(simulated[scenario], mc); });
   std::error_code ec;
   fs::remove_all(work, ec);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
