@@ -12,6 +12,7 @@
 #include "core/records.hpp"
 #include "sim/androsensor_writer.hpp"
 #include "sim/sensor_model.hpp"
+#include "temp_dir.hpp"
 
 namespace trenchtrace::calibration::testing {
 
@@ -88,24 +89,15 @@ inline std::string writeAndroSensor(const std::string& path, const std::vector<S
   return path;
 }
 
+// tests/temp_dir.hpp's folder, its path as a string.
 class TempDir {
  public:
-  explicit TempDir(const std::string& name) {
-    std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() / ("trenchtrace-calib-" + name + "-" + std::to_string(rd()));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::string path() const { return path_.string(); }
+  explicit TempDir(const std::string& /*name: the test's, for the reader*/) {}
+  std::string file(const std::string& name) const { return dir_.file(name); }
+  std::string path() const { return dir_.path().string(); }
 
  private:
-  std::filesystem::path path_;
+  trenchtrace::testing::TempDir dir_;
 };
 
 }  // namespace trenchtrace::calibration::testing

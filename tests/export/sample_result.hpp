@@ -10,6 +10,7 @@
 
 #include "core/result.hpp"
 #include "geodesy/frame.hpp"
+#include "temp_dir.hpp"
 
 namespace trenchtrace::exporting::testing {
 
@@ -89,24 +90,6 @@ inline SurveyResult sampleResult() {
 }
 
 // A fresh, empty temporary folder, removed at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() /
-            ("trenchtrace-export-test-" + std::to_string(rd()) + std::to_string(rd()));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+using trenchtrace::testing::TempDir;
 
 }  // namespace trenchtrace::exporting::testing

@@ -10,30 +10,22 @@
 #include <unistd.h>
 
 #include "sim/simulator.hpp"
+#include "temp_dir.hpp"
 
 namespace trenchtrace::sim::testing {
 
 inline std::string wmmPath() { return TRENCHTRACE_SHARED_DIR "/data/wmm/WMM2025.COF"; }
 
-// A folder of its own for one test, emptied first and removed when the test ends.
+// A folder of its own for one test (tests/temp_dir.hpp), removed when the test ends; a string,
+// as the simulator takes its output folder.
 class TempDir {
  public:
-  explicit TempDir(const std::string& name)
-      : path_((std::filesystem::temp_directory_path() /
-               ("trenchtrace_sim_" + name + "_" + std::to_string(::getpid())))
-                  .string()) {
-    std::filesystem::remove_all(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
+  explicit TempDir(const std::string& /*name: the test's, for the reader*/) : path_(dir_.path().string()) {}
   const std::string& path() const { return path_; }
   operator const std::string&() const { return path_; }
 
  private:
+  trenchtrace::testing::TempDir dir_;
   std::string path_;
 };
 
