@@ -105,12 +105,6 @@ std::string polyline(const std::vector<std::pair<double, double>>& pts, const st
   return s + "/>\n";
 }
 
-const StationResult* findStation(const SurveyResult& r, const std::string& id) {
-  for (const auto& s : r.stations)
-    if (s.id == id) return &s;
-  return nullptr;
-}
-
 // ---- the trace plot --------------------------------------------------------------------------
 
 std::string tracePlot(const SurveyResult& r, const ReportExtras& x) {

@@ -64,5 +64,7 @@ TEST(BestMethod, BeatsTheThesisMethodAndItsBoundsHold) {
   EXPECT_GE(best.within_xy / n, 0.95);
   EXPECT_GE(best.within_z / n, 0.95);
   // Of the epochs claimed class A, at most 5 % are not.
-  if (best.claimed_a > 0) EXPECT_LE(static_cast<double>(best.false_a) / best.claimed_a, 0.05);
+  if (best.claimed_a > 0) {
+    EXPECT_LE(static_cast<double>(best.false_a) / best.claimed_a, 0.05);
+  }
 }
