@@ -117,6 +117,7 @@ std::string planJson(const PlanRequest& plan, const KnownPointAdvice& advice) {
   j["calibration"] = {{"sigma_heading_offset_deg", plan.spec.calibration.heading_offset_sigma_deg},
                       {"sigma_heading_scale", plan.spec.calibration.heading_scale_sigma},
                       {"sigma_step_scale", plan.spec.calibration.step_model_sigma}};
+  j["known_point_accuracy"] = {{"sigma_xy_m", plan.spec.control.sigma_xy_m}, {"sigma_H_m", plan.spec.control.sigma_H_m}};
   j["as_planned"] = predictionJson(advice.as_planned);
   j["advice"] = {{"max_known_points", plan.max_added_known_points},
                  {"class_a_everywhere", advice.class_a_everywhere}, {"add_known_points", ojson::array()}};

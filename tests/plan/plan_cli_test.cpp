@@ -52,6 +52,7 @@ TEST_F(PlanCli, ExamplePlanWritesThePredictionAndTheAdvice) {
   EXPECT_NE(r.output.find("advice: add known points"), std::string::npos) << r.output;
   std::ifstream in(dir_ / "out" / "plan.json");
   const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_DOUBLE_EQ(j.at("known_point_accuracy").at("sigma_H_m").get<double>(), 0.01);  // the plan's own
   const auto& stations = j.at("as_planned").at("stations");
   ASSERT_EQ(stations.size(), 5u);  // S0 .. S4, out and back
   EXPECT_TRUE(stations[0].at("known").get<bool>());
