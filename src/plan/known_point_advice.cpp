@@ -26,9 +26,10 @@ bool better(const Prediction& a, const Prediction& b) {
 
 KnownPointAdvice adviseKnownPoints(const PlanRequest& plan, const std::function<void(int, int)>& progress) {
   KnownPointAdvice advice;
-  advice.as_planned = predictSurvey(plan.spec, plan.flexible_network);
+  PlannedRun run(plan.spec, plan.flexible_network);
+  advice.as_planned = run.predict();
   advice.with_advice = advice.as_planned;
-  sim::SimulationSpec current = plan.spec;
+  std::vector<std::string> added_ids;
   int done = 0;
   for (int added = 0; added < plan.max_added_known_points && !advice.with_advice.allStationsClassA(); ++added) {
     const int candidates = unknownStations(advice.with_advice);
@@ -38,16 +39,14 @@ KnownPointAdvice adviseKnownPoints(const PlanRequest& plan, const std::function<
     std::string best_id;
     for (const auto& station : advice.with_advice.stations) {
       if (station.known) continue;
-      sim::SimulationSpec trial = current;
-      for (auto& s : trial.route.stations)
-        if (s.id == station.id) s.known = true;
-      const Prediction p = predictSurvey(trial, plan.flexible_network);
+      std::vector<std::string> trial = added_ids;
+      trial.push_back(station.id);
+      const Prediction p = run.predict(trial);
       if (progress) progress(++done, total);
       if (better(p, best_trial)) best_trial = p, best_id = station.id;
     }
     if (best_id.empty()) break;  // no single station helps
-    for (auto& s : current.route.stations)
-      if (s.id == best_id) s.known = true;
+    added_ids.push_back(best_id);
     advice.steps.push_back({best_id, stationsClassA(best_trial), best_trial.worstStationBound95Xy_m()});
     advice.with_advice = best_trial;
   }

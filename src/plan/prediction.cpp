@@ -94,19 +94,53 @@ sim::SimulationSpec withoutRandomErrors(sim::SimulationSpec spec) {
   return spec;
 }
 
-Prediction predictSurvey(const sim::SimulationSpec& planned, bool flexible_network) {
-  const TemporaryFolder folder;
-  const sim::SimulationSpec spec = withoutRandomErrors(planned);
-  const sim::SimulationOutput run = sim::simulateSurvey(spec, folder.path().string());
-  Survey survey = io::readSurveyFile(run.survey_json);
-  survey.flexible_network = flexible_network;
-  const std::vector<sim::TruthSample> truth = sim::readTruthCsv(run.truth_csv);
-  const pipeline::PreparedSurvey prepared = pipeline::prepareSurvey(survey);
+struct PlannedRun::State {
+  sim::SimulationSpec planned;
+  bool flexible_network = false;
+  double duration_s = 0;
+  Survey survey;  // prepared.survey points here: its known flags are what predict() changes
+  std::vector<sim::TruthSample> truth;
+  pipeline::PreparedSurvey prepared;
+};
+
+PlannedRun::PlannedRun(const sim::SimulationSpec& planned, bool flexible_network) : state_(std::make_unique<State>()) {
+  State& st = *state_;
+  st.planned = planned;
+  st.flexible_network = flexible_network;
+  const TemporaryFolder folder;  // everything is read before it goes
+  const sim::SimulationOutput run = sim::simulateSurvey(withoutRandomErrors(planned), folder.path().string());
+  st.duration_s = run.duration_s;
+  st.survey = io::readSurveyFile(run.survey_json);
+  st.survey.flexible_network = flexible_network;
+  st.truth = sim::readTruthCsv(run.truth_csv);
+  st.prepared = pipeline::prepareSurvey(st.survey);
+}
+
+PlannedRun::~PlannedRun() = default;
+
+Prediction PlannedRun::predict(const std::vector<std::string>& also_known) {
+  State& st = *state_;
+  const sim::SimulationSpec& planned = st.planned;
+  const bool flexible_network = st.flexible_network;
+  const auto isKnown = [&](const std::string& id) {
+    return planned.route.station(id).known || std::find(also_known.begin(), also_known.end(), id) != also_known.end();
+  };
+  // The known points at their planned (true) coordinates with the plan's stated accuracy. The
+  // dead reckoning's start stays where the one preparation put it: on the first station, known
+  // or (without errors) its GNSS position, the same point.
+  for (Station& station : st.survey.stations) {
+    station.known.reset();
+    if (!isKnown(station.id)) continue;
+    const sim::RouteStation& rs = planned.route.station(station.id);
+    station.known = KnownPoint{rs.E_m, rs.N_m, rs.H_m, planned.control.sigma_xy_m, planned.control.sigma_H_m};
+  }
+  const pipeline::PreparedSurvey& prepared = st.prepared;
+  const std::vector<sim::TruthSample>& truth = st.truth;
   const pipeline::MethodOutput best = pipeline::runBestMethod(prepared);
 
   Prediction out;
   out.name = planned.name;
-  out.duration_s = run.duration_s;
+  out.duration_s = st.duration_s;
   for (const auto& leg : prepared.track.legs) out.walked_m += leg.distance_m;
   out.warnings = best.warnings;
   for (const auto& [key, value] : best.parameters)
@@ -152,7 +186,7 @@ Prediction predictSurvey(const sim::SimulationSpec& planned, bool flexible_netwo
     if (std::any_of(out.stations.begin(), out.stations.end(), [&](const auto& s) { return s.id == id; })) continue;
     const sim::RouteStation& rs = planned.route.station(id);
     StationPrediction sp;
-    sp.id = id, sp.known = rs.known, sp.E_m = rs.E_m, sp.N_m = rs.N_m, sp.H_m = rs.H_m;
+    sp.id = id, sp.known = isKnown(id), sp.E_m = rs.E_m, sp.N_m = rs.N_m, sp.H_m = rs.H_m;
     const auto it = best.stations.find(id);
     if (it != best.stations.end()) {
       const pipeline::Covariance3& P = it->second.P_m2;
@@ -165,6 +199,10 @@ Prediction predictSurvey(const sim::SimulationSpec& planned, bool flexible_netwo
     out.stations.push_back(sp);
   }
   return out;
+}
+
+Prediction predictSurvey(const sim::SimulationSpec& planned, bool flexible_network) {
+  return PlannedRun(planned, flexible_network).predict();
 }
 
 }  // namespace trenchtrace::plan

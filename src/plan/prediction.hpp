@@ -7,6 +7,7 @@
 // geometry and on the stated uncertainties, not on the errors drawn: so this one run gives the
 // covariance every real run of the plan would report, and from it the distribution of the errors
 // to expect (plan/error_distribution.hpp). bench/plan checks the prediction against Monte-Carlo.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,23 @@ double informationEquivalentReportFactor(const sim::GnssErrorSpec& gnss, double 
 
 // The spec with every random error switched off (what predictSurvey simulates).
 sim::SimulationSpec withoutRandomErrors(sim::SimulationSpec spec);
+
+// One run of a plan without random errors, simulated and prepared once, that `best` processes
+// again with more stations known (the known-point advice's trials): only the survey's known
+// flags change between predictions, so only the adjustment runs again. Throws as predictSurvey.
+class PlannedRun {
+ public:
+  explicit PlannedRun(const sim::SimulationSpec& planned, bool flexible_network = false);
+  ~PlannedRun();
+  PlannedRun(const PlannedRun&) = delete;
+  PlannedRun& operator=(const PlannedRun&) = delete;
+  // The prediction with the plan's known stations and `also_known` (station ids) known.
+  Prediction predict(const std::vector<std::string>& also_known = {});
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // Simulates `planned` without random errors in a temporary folder (removed after), processes it
 // with `best`. Throws ConfigError for a route the simulator cannot walk, ProcessingError when

@@ -100,6 +100,22 @@ TEST_F(Prediction, AKnownPointsStatedAccuracyIsInTheHeightsBounds) {
   EXPECT_NEAR(a.p95_xy_m, b.p95_xy_m, 0.01);  // heights only
 }
 
+TEST_F(Prediction, ARunProcessedAgainWithMoreKnownPointsIsTheSameAsSimulatingThem) {
+  sim::SimulationSpec spec = sim::namedScenario("long-500", 1), with_g2 = spec;
+  for (auto& s : with_g2.route.stations)
+    if (s.id == "G2") s.known = true;
+  plan::PlannedRun run(spec);
+  const plan::Prediction as_planned = run.predict(), reprocessed = run.predict({"G2"});
+  const plan::Prediction simulated = plan::predictSurvey(with_g2);
+  EXPECT_TRUE(station(reprocessed, "G2").known);
+  EXPECT_LT(reprocessed.p95_xy_m, 0.7 * as_planned.p95_xy_m);  // a known point mid-route helps
+  EXPECT_NEAR(reprocessed.p95_xy_m, simulated.p95_xy_m, 1e-3);
+  EXPECT_NEAR(reprocessed.p95_z_m, simulated.p95_z_m, 1e-3);
+  for (const auto& s : simulated.stations) EXPECT_NEAR(station(reprocessed, s.id).bound95_xy_m, s.bound95_xy_m, 1e-3) << s.id;
+  // The run is not changed by a trial: the plan as planned again.
+  EXPECT_NEAR(run.predict().p95_xy_m, as_planned.p95_xy_m, 1e-9);
+}
+
 TEST_F(Prediction, OneKnownPointIsNotClassAFarFromIt) {
   const plan::Prediction p = plan::predictSurvey(plan::planFromScenario("thesis").spec);
   ASSERT_EQ(p.stations.size(), 3u);
