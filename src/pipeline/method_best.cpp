@@ -181,11 +181,14 @@ double meanGyroHeading_rad(const PreparedSurvey& p, std::size_t from, const pdr:
 // recorded azimuth in [0, 360)) cannot tell two magnetic headings (1 - scale) x 360 deg apart
 // just west of north: a walk there may be read on either side of the gap. The gyroscope tells
 // which: the walk's mean heading is the walk before's plus what the gyroscope turned between
-// the two walks' means (their wobble cancels). Returns, per leg, whether it was so decided
-// (the first walk has none before it).
-std::vector<bool> resolveNorthAmbiguity(const PreparedSurvey& p, const WalkStructure& w,
-                                        std::vector<estimate::AdjustmentLeg>& legs, std::vector<std::string>& warnings) {
-  std::vector<bool> decided(legs.size(), false);
+// the two walks' means (their wobble cancels). Returns, per leg, how its reading stands: clear
+// of the gap, decided so, or left to the network (the first walk has no walk before it; the
+// gyroscope may not tell).
+enum class GapReading { Clear, Decided, Undecided };
+std::vector<GapReading> resolveNorthAmbiguity(const PreparedSurvey& p, const WalkStructure& w,
+                                              std::vector<estimate::AdjustmentLeg>& legs,
+                                              std::vector<std::string>& warnings) {
+  std::vector<GapReading> decided(legs.size(), GapReading::Clear);
   const double scale = p.survey->heading_scale;
   if (scale >= 1.0 || legs.empty()) return decided;
   const double zone_deg = pdr::headingGapZone_deg(scale, p.survey->sigma_heading_scale);
@@ -204,6 +207,7 @@ std::vector<bool> resolveNorthAmbiguity(const PreparedSurvey& p, const WalkStruc
   for (std::size_t i = 0; i < legs.size(); ++i) {
     const pdr::MotionSegment& seg = walkSegment(p, w, legs[i]);
     if (!touchesHeadingGap(p, seg, zone_deg)) continue;
+    decided[i] = GapReading::Undecided;
     if (i == 0) continue;  // left to the network (chooseGapReadings)
     const pdr::MotionSegment& before = walkSegment(p, w, legs[i - 1]);
     const double turned = meanGyroHeading_rad(p, before.begin, seg, bias) - meanGyroHeading_rad(p, before.begin, before, bias);
@@ -213,7 +217,7 @@ std::vector<bool> resolveNorthAmbiguity(const PreparedSurvey& p, const WalkStruc
     const double miss_other = std::abs(std::remainder(other.grid_azimuth_rad - predicted, 2 * M_PI));
     // Decided only when one reading is clearly the gyroscope's (the band is 5.7° wide for 0.9843).
     if (std::abs(miss_here - miss_other) < 0.5 * gap_rad) continue;
-    decided[i] = true;
+    decided[i] = GapReading::Decided;
     if (miss_other < miss_here) {
       legs[i] = other;
       warnings.push_back("the walk from stop " + std::to_string(legs[i].from_stop) +
@@ -227,20 +231,15 @@ std::vector<bool> resolveNorthAmbiguity(const PreparedSurvey& p, const WalkStruc
 // Walks that touch the gap and that the gyroscope could not decide (the first walk): each is
 // tried on the other side too, and the reading the whole network fits better (known points, the
 // other walks, GNSS) is kept.
-void chooseGapReadings(const PreparedSurvey& p, const WalkStructure& w, const std::vector<bool>& decided,
+void chooseGapReadings(const PreparedSurvey& p, const std::vector<GapReading>& readings,
                        const std::vector<estimate::AdjustmentStation>& stations,
                        const std::vector<estimate::AdjustmentStop>& stops, std::vector<estimate::AdjustmentLeg>& legs,
                        const std::vector<estimate::AdjustmentEpoch>& epochs,
                        const std::vector<estimate::TurnScaleObservation>& turns, const estimate::AdjustmentModel& model,
                        estimate::AdjustmentResult& r, std::vector<std::string>& warnings) {
-  const double scale = p.survey->heading_scale;
-  if (scale >= 1.0) return;
-  const double zone_deg = pdr::headingGapZone_deg(scale, p.survey->sigma_heading_scale);
-  const double gap_rad = 2.0 * M_PI * (1.0 - scale);
+  const double gap_rad = 2.0 * M_PI * (1.0 - p.survey->heading_scale);
   for (std::size_t i = 0; i < legs.size(); ++i) {
-    if (decided[i]) continue;
-    const pdr::MotionSegment& seg = walkSegment(p, w, legs[i]);
-    if (!touchesHeadingGap(p, seg, zone_deg)) continue;
+    if (readings[i] != GapReading::Undecided) continue;
     auto trial = legs;
     trial[i] = otherSideOfGap(legs[i], gap_rad);
     estimate::AdjustmentResult alternative = estimate::adjustNetwork(stations, stops, trial, epochs, turns, model);
@@ -277,7 +276,7 @@ void recommendKnownPoint(const WalkStructure& w, const std::vector<estimate::Adj
   for (std::size_t j = 0; j < stations.size(); ++j) {
     if (stations[j].known) continue;
     auto trial = stations;
-    trial[j] = {true, r.stations[j].E_m, r.stations[j].N_m, 0.02};
+    trial[j] = {true, r.stations[j].E_m, r.stations[j].N_m, KnownPoint{}.sigma_xy_m};  // a surveyed point
     const double t = worstBound_m(estimate::adjustNetwork(trial, stops, legs, epochs, turns, model), trial);
     if (t < best_worst) best_worst = t, best_j = j;
   }
@@ -365,7 +364,7 @@ MethodOutput runBestMethod(const PreparedSurvey& p, const BestOptions& options) 
     leg.sigma_azimuth_rad = options.walk.azimuth_deg * kDegToRad;
     legs.push_back(leg);
   }
-  const std::vector<bool> gap_decided = resolveNorthAmbiguity(p, w, legs, out.warnings);
+  const std::vector<GapReading> gap_readings = resolveNorthAmbiguity(p, w, legs, out.warnings);
   std::vector<estimate::AdjustmentEpoch> epochs;
   for (std::size_t e = 0; e < p.epochs.size(); ++e) {
     estimate::AdjustmentEpoch a;
@@ -388,7 +387,7 @@ MethodOutput runBestMethod(const PreparedSurvey& p, const BestOptions& options) 
   model.sigma_step_scale = survey.sigma_step_scale;
   const std::vector<estimate::TurnScaleObservation> turns = turnObservations(p);
   estimate::AdjustmentResult r = estimate::adjustNetwork(stations, stops, legs, epochs, turns, model);
-  chooseGapReadings(p, w, gap_decided, stations, stops, legs, epochs, turns, model, r, out.warnings);
+  chooseGapReadings(p, gap_readings, stations, stops, legs, epochs, turns, model, r, out.warnings);
   recommendKnownPoint(w, stations, stops, legs, epochs, turns, model, r, survey.flexible_network, out.warnings);
 
   for (std::size_t e = 0; e < p.epochs.size(); ++e) {
