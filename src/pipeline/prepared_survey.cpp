@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include "core/errors.hpp"
 #include "io/recording.hpp"
@@ -35,6 +37,32 @@ io::HeadingReference readRecordings(const Survey& survey, PreparedSurvey& out, s
     throw ProcessingError(survey.file + ": no motion sensor recording among the inputs");
   if (fixes.empty()) throw ProcessingError(survey.file + ": no GNSS fix among the inputs");
   return aligned.heading_reference;
+}
+
+// Steps are found in the accelerometer at several samples per step (one step is ~0.7 s); a
+// logger set to record motion rarely (GnssLogger's UncalAccel can come once a minute) would
+// otherwise look like one long stop and fail later on a misleading stop count.
+constexpr double kMinMotionRate_Hz = 5.0;
+
+void checkMotionRate(const Survey& survey, const std::vector<SensorSample>& samples) {
+  std::vector<double> intervals_s;
+  const SensorSample* previous = nullptr;
+  for (const SensorSample& s : samples) {
+    if (!isPresent(s.accel_body_mps2.x)) continue;
+    if (previous) intervals_s.push_back(s.time.secondsSince(previous->time));
+    previous = &s;
+  }
+  if (intervals_s.empty()) throw ProcessingError(survey.file + ": no accelerometer sample among the inputs");
+  // The median interval: robust to a gap or a burst.
+  std::nth_element(intervals_s.begin(), intervals_s.begin() + intervals_s.size() / 2, intervals_s.end());
+  const double median_s = intervals_s[intervals_s.size() / 2];
+  if (median_s * kMinMotionRate_Hz <= 1.0) return;
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                ": the accelerometer was recorded at %.3g Hz (%zu samples, one every %.3g s): steps need %.0f Hz "
+                "or more; record the accelerometer, gyroscope and orientation at the logger's fastest rate",
+                1.0 / median_s, intervals_s.size() + 1, median_s, kMinMotionRate_Hz);
+  throw ProcessingError(survey.file + buf);
 }
 
 // The fixes inside the sensor recording, in the output frame. Fixes without a height (an NMEA
@@ -117,6 +145,7 @@ PreparedSurvey prepareSurvey(const Survey& survey, const ProgressFunction& progr
   report(progress, "reading inputs", 0.0);
   std::vector<GnssFix> fixes;
   const io::HeadingReference heading_reference = readRecordings(survey, out, fixes);
+  checkMotionRate(survey, out.samples);
 
   report(progress, "geodesy", 0.2);
   out.frame = geodesy::OutputFrame::create({survey.crs, survey.vertical_crs, survey.geoid_grid});
