@@ -89,7 +89,12 @@ SurveyResult assembleResult(const PreparedSurvey& prepared, const MethodOutput& 
     sr.visits = 1;
     sr.known = st.known.has_value();
     if (st.known) {
-      sr.position = classed({st.known->E_m, st.known->N_m, st.known->H_m, {}}, survey.flexible_network);
+      // The given coordinates, as uncertain as the survey file says they are.
+      const KnownPoint& k = *st.known;
+      PositionEstimate given{k.E_m, k.N_m, k.H_m, {}};
+      given.P_m2[0][0] = given.P_m2[1][1] = k.sigma_xy_m * k.sigma_xy_m;
+      given.P_m2[2][2] = k.sigma_H_m * k.sigma_H_m;
+      sr.position = classed(given, survey.flexible_network);
     } else {
       const auto it = method.stations.find(st.id);
       sr.position = classed(it != method.stations.end() ? it->second : meanOfStops(st.id, prepared, method),

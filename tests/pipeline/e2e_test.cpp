@@ -89,6 +89,16 @@ TEST_F(EndToEnd, ProcessWritesEveryOutputAndTheyParse) {
   ASSERT_TRUE(report.contains("protocol"));
   for (const auto& c : report["protocol"]) EXPECT_TRUE(c["passed"].get<bool>()) << c.dump();
   ASSERT_EQ(report["misclosures"].size(), 2u);  // the start and the end on P0
+  // The known point: its given coordinates with the accuracy survey.json states (2 cm), not zero.
+  const auto result = nlohmann::json::parse(readAll(out / "result.json"));
+  const auto survey = nlohmann::json::parse(readAll(dir() / "survey/survey.json"));
+  const auto& p0 = result["stations"][0];
+  ASSERT_EQ(p0["id"], "P0");
+  EXPECT_TRUE(p0["known"].get<bool>());
+  EXPECT_EQ(p0["position"]["E"], survey["stations"][0]["known"]["E"]);
+  EXPECT_DOUBLE_EQ(p0["position"]["sigma_E"].get<double>(), survey["stations"][0]["known"]["sigma_xy_m"].get<double>());
+  EXPECT_DOUBLE_EQ(p0["position"]["sigma_H"].get<double>(), 0.02);
+  EXPECT_EQ(p0["position"]["class_xy"], "A");
 }
 
 TEST_F(EndToEnd, FusedTraceIsCloserToTruthThanGnssAlone) {
