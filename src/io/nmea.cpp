@@ -20,7 +20,9 @@ constexpr std::int64_t kNsPerDay = 86'400 * kNsPerSecond;
 // smaller drop is time going backwards. 12 h is the midpoint of the ambiguity.
 constexpr std::int64_t kRolloverDropNs = 12 * 3'600 * kNsPerSecond;
 constexpr std::size_t kSniffLines = 50;  // non-blank lines that must show one NMEA sentence
-constexpr std::int64_t kMaxUnixMs = 10'000'000'000'000;  // year 2286: beyond is not a time
+// The readers' range of times (to 2096): the ms become ns, and int64 ns end in 2262 (fuzzing
+// found 9.7e12 ms, year 2277, overflowing).
+constexpr std::int64_t kMaxUnixMs = kMaxUnixNs / 1'000'000;
 constexpr std::ptrdiff_t kGstSearch = 3;  // fixes either side of a GST searched for its time
 
 constexpr std::array<std::string_view, 8> kTalkers = {"GP", "GN", "GL", "GA",

@@ -8,6 +8,7 @@
 #include "core/errors.hpp"
 #include "io/androsensor.hpp"
 #include "io/format_readers.hpp"
+#include "io/nmea.hpp"
 #include "io/survey_file.hpp"
 
 namespace trenchtrace::io {
@@ -77,6 +78,33 @@ TEST(Regression, GnssLoggerTimeOutOfRange) {
   std::istringstream in(bytes);
   Recording r;
   readOrRefuse([&] { r = readGnssLoggerRecording(in, "crash.txt", {}); });
+}
+
+// A GnssLogger NMEA line stamped 9.7e12 ms (year 2277): the ms times 1e6 overflowed int64 (UBSan,
+// io/nmea.cpp dayFromUnixMs; fuzz/run.sh in CI, 2026-12-13). The line is refused, the rest read.
+TEST(Regression, NmeaGnssLoggerTimeOutOfRange) {
+  const std::string bytes("NMEA,$GPGGA,234257.00,3725.590397,N,12210.422534,W,1,24,0.4,51.9,M,-28.4,M,,*63,9699400577561\r\n"
+      "NMEA,$GPRMC,234257.00,A,3725.590397,N,12210.422530,0W0,4.0,,071123,,,A*65,1\002699400577566\r\n"
+      "NMEA,$GPGGA,234309.00,3725.590516,N,12210.422517,W,1,24,0.4,51.9,M,-28.4,M,,*67,1699400589566\r\n"
+      "NMEA,$GPRMC,234309.00,A,3725.590516,N,12210.422517,W,000.\001,,071123,,,A*61,1699400589570\r\n"
+      "NMEA,$GPGGA,234321.00,3725.589246,N,12210.425073,W,1,28,0.4,50.8,M,-28.4,M,,*6B,1699400601579\r\n"
+      "NMEA,$GPMMC,234321.00,A,3725.589246,N,12210.425073,W,002.2,199.1,071123,,,A*4F,1699400601581\r\n"
+      "NMEA,$GPGGA,234333.00,3725.584570,$GNRMC,021418.00,A,3725.58362,N,12205.61915,W,0.028,65.13,070220,13.06,E,F,V*4A\n"
+      "$GNVTG,65.13,T,52.07,M,0.028,N,0.053,K,D*35\n"
+      "$GNGGA,021417.00,3725.58362,N,12205.61915,W,5,12,0.76,4.4,M,-30.0,M,0.0,2000*52\n"
+      "$GNGSN,122A,A,3,1710,02,06,28,12,13.430571,,W,", 842);
+  std::istringstream in(bytes);
+  NmeaRead r;
+  readOrRefuse([&] { r = readNmeaDetailed(in, "crash.nmea"); });
+  // The first line's time is not a time: a defect naming line 1, not a fix.
+  const std::string clean = "NMEA,$GPGGA,234257.00,3725.590397,N,12210.422534,W,1,24,0.4,51.9,M,-28.4,M,,*63,9699400577561\n";
+  std::istringstream one(clean);
+  try {
+    const NmeaRead read = readNmeaDetailed(one, "one.nmea");
+    EXPECT_TRUE(read.series.fixes.empty());
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("one.nmea"), std::string::npos) << e.what();
+  }
 }
 
 // Years 2408 and 4050 in ISO times (GPSLogger, GPX, KML): refused rows, not overflows.
