@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/known_point_accuracy.hpp"
 #include "io/profiles.hpp"
 #include "io/recording.hpp"
 
@@ -90,10 +91,9 @@ KnownPoint knownPoint(const json& j, const std::string& where, const Reader& r) 
   if (!j.is_object()) r.fail(where, "must be an object {\"E\":..,\"N\":..,\"H\":..}");
   r.onlyKeys(j, where, {"E", "N", "H", "sigma_xy_m", "sigma_H_m"});
   KnownPoint k{r.number(j, "E", where), r.number(j, "N", where), r.number(j, "H", where)};
-  // A point known exactly does not exist, and a zero weight would make the adjustment singular.
   for (auto [key, value] : {std::pair{"sigma_xy_m", &k.sigma_xy_m}, std::pair{"sigma_H_m", &k.sigma_H_m}}) {
     *value = r.numberOr(j, key, where, *value);
-    if (!(*value >= 0.0005 && *value <= 100)) r.fail(where + "." + key, "must be a 1-sigma between 0.0005 and 100 m");
+    if (!plausibleKnownPointSigma(*value)) r.fail(where + "." + key, kKnownPointSigmaRange);
   }
   return k;
 }

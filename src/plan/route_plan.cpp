@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/errors.hpp"
+#include "core/known_point_accuracy.hpp"
 
 namespace trenchtrace::plan {
 namespace {
@@ -198,8 +199,7 @@ PlanRequest fromLegs(const json& root, const Reader& r, const std::string& base_
     cs.sigma_xy_m = r.number(k, "sigma_xy_m", "known_point_accuracy.", cs.sigma_xy_m);
     cs.sigma_H_m = r.number(k, "sigma_H_m", "known_point_accuracy.", cs.sigma_H_m);
     for (auto [key, value] : {std::pair{"sigma_xy_m", cs.sigma_xy_m}, std::pair{"sigma_H_m", cs.sigma_H_m}})
-      if (!(value >= 0.0005 && value <= 100))
-        r.fail(std::string("known_point_accuracy.") + key, "must be a 1-sigma between 0.0005 and 100 m");
+      if (!plausibleKnownPointSigma(value)) r.fail(std::string("known_point_accuracy.") + key, kKnownPointSigmaRange);
   }
   readPlanOptions(root, r, plan);
   return plan;

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/errors.hpp"
+#include "core/known_point_accuracy.hpp"
 #include "geodesy/magnetic.hpp"
 #include "sim/androsensor_writer.hpp"
 #include "sim/nmea_writer.hpp"
@@ -36,7 +37,7 @@ void checkSpec(const SimulationSpec& spec) {
     throw ConfigError("simulation: heading offset_max_deg is below offset_min_deg");
   // The survey reader's range for a known point's stated sigma.
   for (const double sigma : {spec.control.sigma_xy_m, spec.control.sigma_H_m})
-    if (!(sigma >= 0.0005 && sigma <= 100)) throw ConfigError("simulation: control sigmas must be 0.0005 to 100 m");
+    if (!plausibleKnownPointSigma(sigma)) throw ConfigError(std::string("simulation: control sigmas ") + kKnownPointSigmaRange);
   std::set<std::string> ids;
   for (const RouteStation& s : spec.route.stations)
     if (!ids.insert(s.id).second) throw ConfigError("simulation: station '" + s.id + "' defined twice");
